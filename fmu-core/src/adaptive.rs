@@ -54,6 +54,11 @@ pub const RETRY: u32 = 64;
 /// step with `limit_torque`), far less than a sliding mode would.
 pub const BUDGET: u32 = 4;
 
+/// A fallback substep whose state moved by more than this fraction of its scale (the state's
+/// nominal plus its size) away from the trapezoid of its end slopes is no approximation of the
+/// solution but the fixed method's instability: a mode too stiff for the substep.
+const FALLBACK_DEFECT: f64 = 1e-2;
+
 /// What the error-controlled step did, for the benchmarks and tests.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub struct StepStats {
@@ -171,13 +176,26 @@ pub(crate) fn advance<O: Observer, const K: u8>(
     let atol = nominal(p) * p.abs_tol;
     let fixed_cost =
         4 * integrator::substeps(h, p.max_internal_step).min(u64::from(u32::MAX / 32)) as u32 + 1;
-    let budget = BUDGET * fixed_cost;
+    let mut budget = BUDGET * fixed_cost;
     if ctrl.h.is_nan() || ctrl.h <= 0.0 {
         ctrl.h = p.max_internal_step;
     }
+    if f.castor() {
+        // Free castor has no sliding mode (no controller, no valve, no supply), and its
+        // bypass stiffens as (A r)²: past about 250 cm² the fixed substeps are unstable there
+        // (docs/model.md §8.2). The error-controlled method takes the whole step.
+        ctrl.skip = 0;
+        budget = u32::MAX;
+    }
     if ctrl.skip > 0 {
         ctrl.skip -= 1;
-        return Ok(fallback(f, p, 0.0, h, x, k1, out, w));
+        match guarded_fallback(f, p, 0.0, h, x, k1, out, w) {
+            Some(end) => return Ok(end),
+            None => {
+                ctrl.skip = 0;
+                budget = u32::MAX;
+            }
+        }
     }
     let mut t = 0.0;
     let mut rejected_last = false;
@@ -185,8 +203,15 @@ pub(crate) fn advance<O: Observer, const K: u8>(
     let mut last_err = f64::NAN;
     while t < h {
         if w.stats.evaluations > budget {
-            ctrl.skip = RETRY - 1;
-            return Ok(fallback(f, p, t, h, x, k1, out, w));
+            match guarded_fallback(f, p, t, h, x, k1, out, w) {
+                Some(end) => {
+                    ctrl.skip = RETRY - 1;
+                    return Ok(end);
+                }
+                // The fixed substeps are unstable here (a mode stiffer than they can take):
+                // the error-controlled method goes on, at whatever it costs.
+                None => budget = u32::MAX,
+            }
         }
         let remaining = h - t;
         let mut hh = ctrl.h.min(p.max_step);
@@ -260,8 +285,39 @@ fn tolerance_not_met(p: &Params, time: f64, step: f64, error: f64) -> StepError 
     }
 }
 
+/// [`fallback`], undone when a substep is unstable or the end non-finite: the fixed substeps
+/// cannot take a mode much stiffer than `1 / max_internal_step`, and there the
+/// error-controlled method, whose step size follows the stability limit, must go on instead. The peaks, the validity record and the counts are restored; `None`
+/// says the fallback was refused. (An observer of the step has seen the refused points.)
+#[allow(clippy::too_many_arguments)]
+fn guarded_fallback<O: Observer, const K: u8>(
+    f: &StepRhs<'_, O, K>,
+    p: &Params,
+    t: f64,
+    h: f64,
+    x: State,
+    k1: State,
+    out: Outputs,
+    w: &mut Walk<'_>,
+) -> Option<(State, State, Outputs)> {
+    let (peaks, tracker, stats) = (*w.peaks, *w.tracker, *w.stats);
+    let (end, stable) = fallback(f, p, t, h, x, k1, out, w);
+    if stable && end.0.iter().all(|v| v.is_finite()) && end.2.first_non_finite().is_none() {
+        return Some(end);
+    }
+    *w.peaks = peaks;
+    *w.tracker = tracker;
+    // The refused substeps' evaluations still count (they were made).
+    let spent = w.stats.evaluations;
+    *w.stats = stats;
+    w.stats.evaluations = spent;
+    None
+}
+
 /// The rest of the communication step, from local time `t` to `h`, in the fixed RK4
-/// substeps of `integrator` = 0 (at most `max_internal_step`), with the points at their ends.
+/// substeps of `integrator` = 0 (at most `max_internal_step`), with the points at their ends;
+/// and whether every substep stayed within [`FALLBACK_DEFECT`] of the trapezoid of its end
+/// slopes (false: the substeps are unstable here).
 #[allow(clippy::too_many_arguments)]
 fn fallback<O: Observer, const K: u8>(
     f: &StepRhs<'_, O, K>,
@@ -272,14 +328,24 @@ fn fallback<O: Observer, const K: u8>(
     mut k1: State,
     mut out: Outputs,
     w: &mut Walk<'_>,
-) -> (State, State, Outputs) {
+) -> ((State, State, Outputs), bool) {
     let remaining = h - t;
     let n = integrator::substeps(remaining, p.max_internal_step);
     let hs = remaining / n as f64;
+    let scale = nominal(p);
+    let mut stable = true;
     f.observer.every_fourth_eval_is_a_point();
     for i in 0..n {
         let ti = t + i as f64 * hs;
         let (x_new, k_end, out_end) = integrator::rk4_step(f, ti, &x, &k1, hs);
+        stable &= (0..N_STATES).all(|j| {
+            let defect = x_new[j] - x[j] - 0.5 * hs * (k1[j] + k_end[j]);
+            defect.abs() <= FALLBACK_DEFECT * (scale[j] + x[j].abs())
+        });
+        if !stable {
+            w.stats.evaluations += 4 * (i + 1) as u32;
+            return ((x_new, k_end, out_end), false);
+        }
         x = x_new;
         k1 = k_end;
         out = out_end;
@@ -292,7 +358,7 @@ fn fallback<O: Observer, const K: u8>(
     }
     w.stats.rk4_substeps += n as u32;
     w.stats.evaluations += 4 * n as u32;
-    (x, k1, out)
+    ((x, k1, out), true)
 }
 
 /// The right-hand side of the step, keeping the largest `|flow_rate|` and `supply_flow` of

@@ -689,6 +689,11 @@ pub(crate) struct StepRhs<'a, O, const K: u8> {
 }
 
 impl<O: Observer, const K: u8> StepRhs<'_, O, K> {
+    /// Whether the step runs in free castor.
+    pub(crate) fn castor(&self) -> bool {
+        self.u.castor()
+    }
+
     /// The speed at local time `t`, as [`Inputs::ramped`] has it.
     #[inline(always)]
     pub(crate) fn vx_at(&self, t: f64) -> f64 {

@@ -78,9 +78,13 @@ fn bad_inputs_and_step_sizes_change_nothing() {
 
 #[test]
 fn a_diverging_step_is_refused_and_leaves_the_state() {
-    // A substep far beyond the gear's stability limit blows RK4 up; the model refuses the step
-    // rather than storing inf/NaN.
-    let mut m = step5(Params::DEFAULT, 1e-3, 1.2);
+    // A substep far beyond the gear's stability limit blows the fixed RK4 (integrator = 0) up;
+    // the model refuses the step rather than storing inf/NaN.
+    let rk4 = Params {
+        integrator: 0,
+        ..Params::DEFAULT
+    };
+    let mut m = step5(rk4, 1e-3, 1.2);
     m.params.max_internal_step = 10.0;
     let before = m.clone();
     let mut refused = false;
@@ -98,6 +102,27 @@ fn a_diverging_step_is_refused_and_leaves_the_state() {
     assert!(m.state().iter().all(|v| v.is_finite()));
     assert!(m.outputs().first_non_finite().is_none());
     assert!(m.time() >= before.time());
+}
+
+#[test]
+fn the_error_controlled_integrator_refuses_an_unstable_fallback() {
+    // The same 10 s steps with integrator = 1: its fallback to the fixed substeps (10 s each)
+    // would diverge as above; it is undone and the error-controlled method, whose step follows
+    // the stability limit, takes the steps, so they succeed and stay finite. The command is
+    // tracked to its 5° in the end.
+    let mut m = step5(Params::DEFAULT, 1e-3, 1.2);
+    m.params.max_internal_step = 10.0;
+    for _ in 0..3 {
+        m.do_step(10.0).unwrap();
+    }
+    assert!(m.state().iter().all(|v| v.is_finite()));
+    let out = m.outputs();
+    assert!(out.first_non_finite().is_none());
+    assert!(
+        (out.steer_angle - 5.0 * DEG).abs() < 1e-3 * DEG,
+        "{}",
+        out.steer_angle
+    );
 }
 
 #[test]

@@ -11,10 +11,12 @@
 //! - `initializationMode`: after `fmi2SetupExperiment` and `fmi2EnterInitializationMode`.
 //! - `stepComplete`: after `fmi2ExitInitializationMode`, and after every OK step.
 //! - `stepFailed`: after an `fmi2DoStep` that returned `fmi2Discard`. The FMU discards a step
-//!   that would make a state non-finite (docs/model.md, "Integration"). With the fixed parameter
-//!   `max_internal_step` set to 5 s in initialization mode, RK4 is far outside its stability
-//!   region for the ~1000 rad/s steering loop, and with a steer command the state overflows
-//!   within a few 50 s steps; the step that would overflow is discarded.
+//!   that would make a state non-finite (docs/model.md, "Integration"). With the fixed
+//!   parameters `integrator` = 0 (the fixed RK4 substeps; the error-controlled one follows
+//!   the stability limit by itself) and `max_internal_step` = 5 s set in initialization mode,
+//!   RK4 is far outside its stability region for the ~1000 rad/s steering loop, and with a
+//!   steer command the state overflows within a few 50 s steps; the step that would overflow
+//!   is discarded.
 //! - `terminated`: after `fmi2Terminate`.
 //! - `stepInProgress` and `stepCanceled`: unreachable. This FMU steps synchronously
 //!   (`canRunAsynchronuously="false"`): `fmi2DoStep` never returns `fmi2Pending`, so no step is
@@ -245,6 +247,7 @@ struct Vrs {
     fault: fmi2ValueReference,
     kp: fmi2ValueReference,
     max_internal_step: fmi2ValueReference,
+    integrator: fmi2ValueReference,
     steer_angle: fmi2ValueReference,
     slip_angle_nose: fmi2ValueReference,
 }
@@ -258,6 +261,7 @@ impl Vrs {
             fault: fmu.vr("fault"),
             kp: fmu.vr("kp"),
             max_internal_step: fmu.vr("max_internal_step"),
+            integrator: fmu.vr("integrator"),
             steer_angle: fmu.vr("steer_angle"),
             slip_angle_nose: fmu.vr("slip_angle_nose"),
         }
@@ -285,6 +289,7 @@ fn reach<'a>(fmu: &'a Fmu, v: &Vrs, state: State, name: &str, logging_on: bool) 
     if state == StepFailed {
         // A fixed parameter, so set before initialization ends; and a command, so that the
         // unstable integration has something to amplify.
+        assert_eq!(inst.set_integer(v.integrator, 0), fmi2Status::OK);
         assert_eq!(inst.set_real(v.max_internal_step, 5.0), fmi2Status::OK);
         assert_eq!(inst.set_real(v.handwheel_cmd, 0.1), fmi2Status::OK);
     }
@@ -308,7 +313,7 @@ fn reach<'a>(fmu: &'a Fmu, v: &Vrs, state: State, name: &str, logging_on: bool) 
                     ),
                 }
             }
-            panic!("no fmi2Discard after 50 steps of {h} s with max_internal_step = 5 s");
+            panic!("no fmi2Discard after 50 steps of {h} s with integrator 0, max_internal_step = 5 s");
         }
         s => panic!("state {s:?} is not reachable"),
     }

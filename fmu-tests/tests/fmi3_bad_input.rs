@@ -581,12 +581,13 @@ fn steps_past_a_defined_stop_time_are_errors_rounding_is_not() {
 
 #[test]
 fn a_discarded_step_leaves_the_fmu_as_before_in_step_mode() {
-    // With max_internal_step = 5 s the RK4 integration of the ~1000 rad/s loop is unstable and
+    // With integrator = 0 and max_internal_step = 5 s the RK4 integration of the ~1000 rad/s loop is unstable and
     // overflows within a few 50 s steps; the step that would overflow is discarded. FMI 3.0:
     // the FMU is then as before the call (no stepFailed state) and may try a shorter step.
     let fmu = load(default_fmu3_path());
     let inst = fmu.instantiate("discard", true).unwrap();
     assert_eq!(inst.enter_initialization(0.0, None), fmi3Status::OK);
+    assert_eq!(inst.set_int(fmu.vr("integrator"), 0), fmi3Status::OK);
     assert_eq!(
         inst.set_real(fmu.vr("max_internal_step"), 5.0),
         fmi3Status::OK

@@ -145,8 +145,9 @@ fn a_step_discarded_with_logging_on_is_logged_in_its_category() {
     let fmu = load(default_fmu_path());
     let inst = fmu.instantiate("discard", true).unwrap();
     inst.enter_initialization(0.0).unwrap();
-    // As in call_sequence.rs: RK4 far outside its stability region overflows, and the step
+    // As in call_sequence.rs: the fixed RK4 substeps (integrator 0) far outside its stability region overflows, and the step
     // that would overflow is discarded.
+    assert_eq!(inst.set_integer(fmu.vr("integrator"), 0), fmi2Status::OK);
     assert_eq!(
         inst.set_real(fmu.vr("max_internal_step"), 5.0),
         fmi2Status::OK

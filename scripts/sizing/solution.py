@@ -308,8 +308,9 @@ def _phase_detail(w, sol: Solution, p, by_id, model):
         diverged = sum(1 for _, v in failed if "non-finite" in v)
         w("Failed in the FMU" + (f" ({diverged} with a step that went non-finite: at a large `piston_area` the "
                                  "castor bypass's time constant C castor_damping/(A r)² falls below the stability "
-                                 "limit of the RK4 substep, docs/model.md §6.3; halve `max_internal_step` for "
-                                 "these cases to search above it)" if diverged else "") + ":")
+                                 "limit of the RK4 substep, docs/model.md §6.3; with `integrator` = 0 halve "
+                                 "`max_internal_step` for these cases to search above it, or run them with "
+                                 "`integrator` = 1, which leaves the fixed substeps there, §8.2)" if diverged else "") + ":")
         w("")
         w("| case | message |")
         w("|---|---|")
@@ -424,7 +425,8 @@ def _design(w, sol: Solution, cases):
         w(f"{_n(len(errors), 'case')} failed in the FMU there ({_ids(errors)}); the first said: "
           f"{why.replace('|', '/')}. "
           "A step that goes non-finite at a large area is the stiffness limit of docs/model.md §6.3 (the castor "
-          "bypass's time constant falls as 1/(A r)²): halve `max_internal_step` for such cases.")
+          "bypass's time constant falls as 1/(A r)²): with `integrator` = 0 halve `max_internal_step` for such "
+          "cases, or run them with `integrator` = 1 (docs/model.md §8.2).")
     w("")
     if ok:
         def top(key):
