@@ -268,8 +268,18 @@ impl Model {
     }
 
     /// Outputs for the current state and inputs.
+    ///
+    /// Right after a step with held inputs this is the step's own end evaluation (the same
+    /// function at the same state and inputs, so the same numbers) and costs no evaluation.
     pub fn outputs(&self) -> Outputs {
-        evaluate(&self.params, &self.inputs, &self.x).1
+        match &self.end_eval {
+            Some(e) if self.params == self.validated && same_inputs(&e.inputs, &self.inputs) => {
+                let mut out = e.out;
+                out.validity = Limits::of(&self.params).check(&Sample::of(&out, self.inputs.vx));
+                out
+            }
+            _ => evaluate(&self.params, &self.inputs, &self.x).1,
+        }
     }
 
     /// State derivative for the current state and inputs.

@@ -313,7 +313,9 @@ fn reach<'a>(fmu: &'a Fmu, v: &Vrs, state: State, name: &str, logging_on: bool) 
                     ),
                 }
             }
-            panic!("no fmi2Discard after 50 steps of {h} s with integrator 0, max_internal_step = 5 s");
+            panic!(
+                "no fmi2Discard after 50 steps of {h} s with integrator 0, max_internal_step = 5 s"
+            );
         }
         s => panic!("state {s:?} is not reachable"),
     }

@@ -14,7 +14,9 @@
 //! `parameters` sets variables of causality `parameter` before initialization; `inputs` gives
 //! each input a program sampled at the start of every communication step: a constant, a
 //! `step` (`from`, default 0, until `t0`, then `value`), a `ramp` (from `from` at `t0` towards
-//! `value` at `rate` > 0, then held), a `schedule` (`at`: increasing times, `values`: the value
+//! `value` at `rate` > 0, then held; given to an FMU with `canInterpolateInputs` as the value
+//! and its rate over the step, `fmi2SetRealInputDerivatives`, so that it ramps within the step
+//! too), a `schedule` (`at`: increasing times, `values`: the value
 //! held from each time on; before the first, the variable's start value), or for a Boolean a
 //! pulse `{"on": t1, "off": t2}` (true for t1 <= t < t2). `stop_time` (default 20 s) must be a
 //! whole number of `step`s (default 1 ms). The id is a non-empty string without quotes, commas
@@ -85,6 +87,16 @@ fn reached(t: f64, t0: f64, h: f64) -> bool {
 }
 
 impl Program {
+    /// For a ramp, its mean rate over the step from `t` (the chord of its values at `t` and
+    /// `t + h`: the ramp itself except in the steps where it starts or ends); `None` for the
+    /// programs whose value jumps.
+    pub fn rate_over(&self, t: f64, h: f64) -> Option<f64> {
+        match self {
+            Program::Ramp { .. } => Some((self.at(t + h, h) - self.at(t, h)) / h),
+            _ => None,
+        }
+    }
+
     /// The value at time `t` of a run with communication step `h`.
     pub fn at(&self, t: f64, h: f64) -> f64 {
         match self {

@@ -87,6 +87,7 @@ struct Functions {
     fmi2SetInteger: fmi2SetIntegerTYPE,
     fmi2SetBoolean: fmi2SetBooleanTYPE,
     fmi2DoStep: fmi2DoStepTYPE,
+    fmi2SetRealInputDerivatives: fmi2SetRealInputDerivativesTYPE,
 }
 
 /// An unpacked and loaded FMU; its directory is removed on drop.
@@ -144,6 +145,7 @@ impl Fmu {
             fmi2SetInteger: sym!(lib, fmi2SetInteger: fmi2SetIntegerTYPE),
             fmi2SetBoolean: sym!(lib, fmi2SetBoolean: fmi2SetBooleanTYPE),
             fmi2DoStep: sym!(lib, fmi2DoStep: fmi2DoStepTYPE),
+            fmi2SetRealInputDerivatives: sym!(lib, fmi2SetRealInputDerivatives: fmi2SetRealInputDerivativesTYPE),
         };
         Ok(Fmu {
             f,
@@ -282,6 +284,23 @@ impl Instance<'_> {
             fmi2Status::OK => Ok(v[0]),
             s => Err(s),
         }
+    }
+
+    /// `fmi2GetBoolean` of several variables into `out` (same length as `vrs`).
+    pub fn get_booleans(&self, vrs: &[fmi2ValueReference], out: &mut [fmi2Boolean]) -> fmi2Status {
+        if vrs.len() != out.len() {
+            return fmi2Status::Error;
+        }
+        // SAFETY: both arrays have `vrs.len()` elements; `self.c` is live.
+        unsafe { (self.fmu.f.fmi2GetBoolean)(self.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr()) }
+    }
+
+    /// `fmi2SetRealInputDerivatives` of order 1 for one continuous Real input: over the next
+    /// steps the FMU ramps it at `rate` (its unit per second) until it is set again.
+    pub fn set_real_input_rate(&self, vr: fmi2ValueReference, rate: f64) -> fmi2Status {
+        let order: fmi2Integer = 1;
+        // SAFETY: one-element arrays; `self.c` is live.
+        unsafe { (self.fmu.f.fmi2SetRealInputDerivatives)(self.c, &vr, 1, &order, &rate) }
     }
 
     /// `fmi2GetBoolean` of one variable.

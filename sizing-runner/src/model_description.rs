@@ -52,6 +52,9 @@ pub struct ModelDescription {
     pub guid: String,
     /// The `modelIdentifier` of `<CoSimulation>`: the binary is `binaries/linux64/<id>.so`.
     pub model_identifier: String,
+    /// `canInterpolateInputs` of `<CoSimulation>`: the FMU takes input rates
+    /// (`fmi2SetRealInputDerivatives`) for its continuous Real inputs.
+    pub can_interpolate_inputs: bool,
     pub vars: Vec<Var>,
     by_name: BTreeMap<String, usize>,
 }
@@ -83,6 +86,13 @@ pub fn parse(xml: &str) -> Result<ModelDescription, String> {
         .co_simulation
         .clone()
         .ok_or("modelDescription.xml has no <CoSimulation modelIdentifier=...>")?;
+    let can_interpolate_inputs = md
+        .document
+        .root
+        .all("CoSimulation")
+        .next()
+        .and_then(|cs| cs.attr("canInterpolateInputs"))
+        .is_some_and(|v| v == "true");
     let vars: Vec<Var> = md
         .variables
         .iter()
@@ -119,6 +129,7 @@ pub fn parse(xml: &str) -> Result<ModelDescription, String> {
         model_name: md.model_name,
         guid: md.guid,
         model_identifier,
+        can_interpolate_inputs,
         vars,
         by_name,
     })
@@ -153,6 +164,12 @@ mod tests {
         assert_eq!(md.guid, "{abc}");
         assert_eq!(md.model_name, "Toy");
         assert_eq!(md.model_identifier, "ToyId");
+        assert!(!md.can_interpolate_inputs);
+        let interpolating = XML.replace(
+            "canHandleVariableCommunicationStepSize=\"true\"",
+            "canInterpolateInputs=\"true\"",
+        );
+        assert!(parse(&interpolating).unwrap().can_interpolate_inputs);
         assert_eq!(md.vars.len(), 4);
         let k = md.get("k").unwrap();
         assert_eq!(

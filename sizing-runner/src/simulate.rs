@@ -28,7 +28,7 @@
 use std::io::Write;
 use std::path::Path;
 
-use fmi_sys::{fmi2Status, fmi2ValueReference};
+use fmi_sys::{fmi2Boolean, fmi2False, fmi2Status, fmi2ValueReference};
 use serde_json::{json, Map, Value};
 
 use crate::case::{bad, Bad, Case};
@@ -162,16 +162,19 @@ const FINALS: [(&str, &str); 11] = [
 
 /// Value references the runner reads, resolved once.
 pub struct Probe {
-    /// steer_angle_ref, steer_angle, steer_rate, flow_rate, slip_angle_nose
-    track: [fmi2ValueReference; 5],
+    /// steer_angle_ref, steer_angle, steer_rate, flow_rate, slip_angle_nose, supply_flow
+    track: [fmi2ValueReference; 6],
     /// `castor_active`, when the FMU has it: flow in free castor is not pump flow.
     castor: Option<fmi2ValueReference>,
-    supply_flow: fmi2ValueReference,
     /// handwheel_limit, pedal_limit: the authority limits of the pilot's command.
     limits: [fmi2ValueReference; 2],
     /// Indices of handwheel_cmd, pedal_cmd, steering_mode and fault among the variables.
     command: [usize; 4],
     booleans: Vec<(String, fmi2ValueReference)>,
+    /// The value references of `booleans`, read in one call.
+    boolean_vrs: Vec<fmi2ValueReference>,
+    /// Where `castor_active` is among `booleans`.
+    castor_index: Option<usize>,
     finals: Vec<(&'static str, fmi2ValueReference)>,
     /// The time series columns: every input and output.
     series: Vec<Var>,
@@ -180,6 +183,12 @@ pub struct Probe {
 impl Probe {
     pub fn new(md: &ModelDescription) -> Result<Probe, String> {
         let vr = |n: &str| md.get(n).map(|v| v.vr);
+        let booleans: Vec<(String, fmi2ValueReference)> = md
+            .vars
+            .iter()
+            .filter(|v| v.causality == "output" && v.ty == Ty::Boolean)
+            .map(|v| (v.name.clone(), v.vr))
+            .collect();
         Ok(Probe {
             track: [
                 vr("steer_angle_ref")?,
@@ -187,9 +196,9 @@ impl Probe {
                 vr("steer_rate")?,
                 vr("flow_rate")?,
                 vr("slip_angle_nose")?,
+                vr("supply_flow")?,
             ],
             castor: vr("castor_active").ok(),
-            supply_flow: vr("supply_flow")?,
             limits: [vr("handwheel_limit")?, vr("pedal_limit")?],
             command: [
                 index(md, "handwheel_cmd")?,
@@ -197,12 +206,9 @@ impl Probe {
                 index(md, "steering_mode")?,
                 index(md, "fault")?,
             ],
-            booleans: md
-                .vars
-                .iter()
-                .filter(|v| v.causality == "output" && v.ty == Ty::Boolean)
-                .map(|v| (v.name.clone(), v.vr))
-                .collect(),
+            booleans: booleans.clone(),
+            boolean_vrs: booleans.iter().map(|(_, vr)| *vr).collect(),
+            castor_index: booleans.iter().position(|(n, _)| n == "castor_active"),
             finals: FINALS
                 .iter()
                 .map(|(key, var)| Ok((*key, vr(var)?)))
@@ -246,6 +252,8 @@ struct Stats {
     settled_supply_flow: f64,
     ever: Vec<bool>,
     always: Vec<bool>,
+    /// The Boolean outputs as last read.
+    now: Vec<fmi2Boolean>,
 }
 
 fn read_real(inst: &Instance, vr: fmi2ValueReference) -> Result<f64, String> {
@@ -278,28 +286,24 @@ impl Stats {
     /// Samples everything (after a step); `settled`: the point lies SETTLE or more after the
     /// last change of an input.
     fn all(&mut self, inst: &Instance, probe: &Probe, t: f64, settled: bool) -> Result<(), String> {
-        let mut v = [0.0; 5];
+        let mut v = [0.0; 6];
         if inst.get_reals(&probe.track, &mut v) != fmi2Status::OK {
             return Err(format!("fmi2GetReal at t = {t}: {}", inst.messages()));
         }
         self.max_err = self.max_err.max((v[0] - v[1]).abs());
         self.max_rate = self.max_rate.max(v[2].abs());
         self.max_slip = self.max_slip.max(v[4].abs());
-        let mut castor = false;
-        for ((e, a), (_, vr)) in self
-            .ever
-            .iter_mut()
-            .zip(&mut self.always)
-            .zip(&probe.booleans)
-        {
-            let b = read_bool(inst, *vr)?;
+        if inst.get_booleans(&probe.boolean_vrs, &mut self.now) != fmi2Status::OK {
+            return Err(format!("fmi2GetBoolean at t = {t}: {}", inst.messages()));
+        }
+        for ((e, a), b) in self.ever.iter_mut().zip(&mut self.always).zip(&self.now) {
+            let b = *b != fmi2False;
             *e |= b;
             *a &= b;
-            castor |= b && Some(*vr) == probe.castor;
         }
+        let castor = probe.castor_index.is_some_and(|i| self.now[i] != fmi2False);
         if settled {
-            let q = read_real(inst, probe.supply_flow)?;
-            self.settled_supply_flow = self.settled_supply_flow.max(q);
+            self.settled_supply_flow = self.settled_supply_flow.max(v[5]);
         }
         if !castor {
             self.peak_flow_engaged = self.peak_flow_engaged.max(v[3].abs());
@@ -355,7 +359,20 @@ pub fn simulate(
         settled_supply_flow: 0.0,
         ever: vec![false; probe.booleans.len()],
         always: vec![true; probe.booleans.len()],
+        now: vec![fmi2False; probe.booleans.len()],
     };
+    // The ramps the FMU interpolates itself (its continuous Real inputs, when it can), with
+    // the rate last given: a ramp fed as held values would be a small command step at every
+    // communication point, each a transient for the FMU's integrator to resolve.
+    let ramped: Vec<bool> = case
+        .inputs
+        .iter()
+        .map(|(i, _)| {
+            let var = &fmu.md.vars[*i];
+            fmu.md.can_interpolate_inputs && var.ty == Ty::Real && var.variability == "continuous"
+        })
+        .collect();
+    let mut rates = vec![0.0f64; case.inputs.len()];
     let mut row = String::new();
     let mut record = |inst: &Instance, t: f64| -> Result<(), String> {
         if let Some(w) = series.as_mut() {
@@ -373,10 +390,10 @@ pub fn simulate(
     for k in 0..case.steps {
         let t = k as f64 * h;
         let mut changed = false;
-        for ((i, p), prev) in case.inputs.iter().zip(last.iter_mut()) {
+        for (j, ((i, p), prev)) in case.inputs.iter().zip(last.iter_mut()).enumerate() {
             let x = p.at(t, h);
+            let var = &fmu.md.vars[*i];
             if x.to_bits() != prev.to_bits() {
-                let var = &fmu.md.vars[*i];
                 if set(&inst, var, x) != fmi2Status::OK {
                     return Err(Failure::step(format!(
                         "setting {} = {x} at t = {t}: {}",
@@ -385,7 +402,22 @@ pub fn simulate(
                     )));
                 }
                 *prev = x;
+                // Setting a value holds it: the FMU's rate of that input is 0 again.
+                rates[j] = 0.0;
                 changed = true;
+            }
+            if let Some(rate) = p.rate_over(t, h).filter(|_| ramped[j]) {
+                if rate.to_bits() != rates[j].to_bits() {
+                    if inst.set_real_input_rate(var.vr, rate) != fmi2Status::OK {
+                        return Err(Failure::step(format!(
+                            "setting der({}) = {rate} at t = {t}: {}",
+                            var.name,
+                            inst.messages()
+                        )));
+                    }
+                    rates[j] = rate;
+                    changed = true;
+                }
             }
         }
         if changed {

@@ -905,6 +905,60 @@ def check_refused(tmp_path, nws_case, name, text, line, field, words):
     assert calls and all(c.endswith(("--check", "--describe")) for c in calls), calls
 
 
+def test_nws_case_gives_a_ramp_its_rate(tmp_path, nws_case, fmu_dir, model_description):
+    """A ramp input is continuous (docs/sizing.md, Case files): nws-case sets its value at each
+    communication point and its rate over the coming step (fmi2SetRealInputDerivatives, the
+    chord where the ramp starts or ends). The same ramp driven through FMPy's FMU2Slave, value
+    and rate at every point, gives the same steer angle at every point; the ramp held over each
+    step (a staircase) lags it by about half a step's worth of command."""
+    from fmpy.fmi2 import FMU2Slave
+
+    h, t0, rate, value, stop = 1e-3, 0.5, math.radians(10.0), math.radians(3.0), 1.5
+    n = round(stop / h)
+    case = {"id": "ramp", "stop_time": stop, "step": h,
+            "inputs": {"handwheel_cmd": {"kind": "ramp", "t0": t0, "value": value, "rate": rate}}}
+    series = tmp_path / "ramp.csv"
+    p = subprocess.run([str(nws_case), "--fmu", str(fmu_path()), "--series", str(series)],
+                       input=json.dumps(case) + "\n", capture_output=True, text=True, timeout=60)
+    assert p.returncode == 0, p.stderr
+    with series.open() as f:
+        rows = list(csv.DictReader(f))
+    assert len(rows) == n + 1
+    runner = [float(r["steer_angle [rad]"]) for r in rows]
+
+    def ramp(t):
+        return 0.0 if t + 1e-6 * h < t0 else min(rate * (t - t0), value)
+
+    vrs = {v.name: v.valueReference for v in model_description.modelVariables}
+
+    def fmpy_run(with_rate: bool) -> list[float]:
+        s = FMU2Slave(guid=model_description.guid, unzipDirectory=fmu_dir,
+                      modelIdentifier=model_description.coSimulation.modelIdentifier,
+                      instanceName="ramp")
+        s.instantiate()
+        s.setupExperiment(startTime=0.0, stopTime=stop)
+        s.enterInitializationMode()
+        s.exitInitializationMode()
+        out = [s.getReal([vrs["steer_angle"]])[0]]
+        for k in range(n):
+            t = k * h
+            s.setReal([vrs["handwheel_cmd"]], [ramp(t)])
+            if with_rate:
+                s.setRealInputDerivatives([vrs["handwheel_cmd"]], [1], [(ramp(t + h) - ramp(t)) / h])
+            s.doStep(currentCommunicationPoint=t, communicationStepSize=h)
+            out.append(s.getReal([vrs["steer_angle"]])[0])
+        s.terminate()
+        s.freeInstance()
+        return out
+
+    smooth, staircase = fmpy_run(True), fmpy_run(False)
+    assert max(abs(a - b) for a, b in zip(runner, smooth)) <= 1e-12
+    # Half a step of a 10°/s command is 8.7e-5 rad; the wheel, which follows the command,
+    # shows it.
+    assert max(abs(a - b) for a, b in zip(staircase, smooth)) > 1e-5
+    assert abs(runner[-1] - value) < math.radians(0.1)
+
+
 def diagnostics(stderr: str) -> list[dict]:
     """nws-case's diagnostics: every stderr line must be one JSON object."""
     return [json.loads(line) for line in stderr.splitlines() if line.strip()]
