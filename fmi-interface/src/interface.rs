@@ -17,6 +17,9 @@ pub struct Interface<'a, M: TableModel> {
     /// The variables, in `<ModelVariables>` order and increasing value reference. The accessors
     /// are not hashed.
     pub variables: &'a [Variable<M>],
+    /// The position of each value reference among `variables` ([`crate::vr_index`]), for
+    /// lookups in constant time; empty: by binary search. Not hashed.
+    pub vr_index: &'a [u16],
     /// The unit definitions.
     pub units: &'a [Unit],
     /// The capability flags (of `<CoSimulation>`).
@@ -39,7 +42,7 @@ impl<M: TableModel> Copy for Interface<'_, M> {}
 impl<M: TableModel> Interface<'_, M> {
     /// The variable with value reference `vr`, if any.
     pub fn by_vr(&self, vr: u32) -> Option<&Variable<M>> {
-        crate::variable::by_vr(self.variables, vr)
+        crate::variable::by_vr_indexed(self.variables, self.vr_index, vr)
     }
 
     /// Whether `vr` is a continuous state or a state derivative of Model Exchange.

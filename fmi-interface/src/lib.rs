@@ -29,8 +29,8 @@ pub use interface::Interface;
 pub use reader::{Document, Element, ModelDescription, ScalarVariable};
 pub use units::Unit;
 pub use variable::{
-    by_name, by_vr, Bound, Causality, Getter, Initial, Kind, Setter, Start, TableModel,
-    Variability, Variable, View,
+    by_name, by_vr, by_vr_indexed, vr_index, vr_index_len, Bound, Causality, Getter, Initial, Kind,
+    Setter, Start, TableModel, Variability, Variable, View,
 };
 pub use xml::fmi2_xml;
 pub use xml_fmi3::fmi3_xml;

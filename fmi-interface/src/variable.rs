@@ -334,6 +334,63 @@ impl<M: TableModel> Variable<M> {
     }
 }
 
+/// The length of a [`vr_index`] of `variables`: one more than their largest value reference.
+pub const fn vr_index_len<M: TableModel>(variables: &[Variable<M>]) -> usize {
+    let mut len = 0;
+    let mut i = 0;
+    while i < variables.len() {
+        let next = variables[i].vr as usize + 1;
+        if next > len {
+            len = next;
+        }
+        i += 1;
+    }
+    len
+}
+
+/// The position of each value reference among `variables` (`u16::MAX` where there is none),
+/// built at compile time for an FMU's table, so that the FMI getters and setters find a
+/// variable in constant time: `static VR_INDEX: [u16; vr_index_len(VARIABLES)] =
+/// vr_index(VARIABLES);`. Panics (at compile time) if `N` is too short or there are more
+/// variables than a `u16` counts.
+pub const fn vr_index<M: TableModel, const N: usize>(variables: &[Variable<M>]) -> [u16; N] {
+    assert!(
+        variables.len() < u16::MAX as usize,
+        "too many variables for a u16 index"
+    );
+    let mut index = [u16::MAX; N];
+    let mut i = 0;
+    while i < variables.len() {
+        let vr = variables[i].vr as usize;
+        assert!(
+            vr < N,
+            "the index is shorter than the largest value reference"
+        );
+        index[vr] = i as u16;
+        i += 1;
+    }
+    index
+}
+
+/// The variable with value reference `vr` in `variables`, by `index` (a [`vr_index`] of them)
+/// where it names it, else by binary search: `variables` are in increasing value reference
+/// (each FMU's tests check it). An index of other variables is never trusted: the entry it
+/// gives must carry `vr`.
+pub fn by_vr_indexed<'v, M: TableModel>(
+    variables: &'v [Variable<M>],
+    index: &[u16],
+    vr: u32,
+) -> Option<&'v Variable<M>> {
+    if let Some(v) = index
+        .get(vr as usize)
+        .and_then(|&i| variables.get(usize::from(i)))
+        .filter(|v| v.vr == vr)
+    {
+        return Some(v);
+    }
+    by_vr(variables, vr)
+}
+
 /// The variable with value reference `vr` in `variables`, which are in increasing value
 /// reference (each FMU's tests check it), found by binary search.
 pub fn by_vr<M: TableModel>(variables: &[Variable<M>], vr: u32) -> Option<&Variable<M>> {

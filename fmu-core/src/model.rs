@@ -273,7 +273,10 @@ impl Model {
     /// function at the same state and inputs, so the same numbers) and costs no evaluation.
     pub fn outputs(&self) -> Outputs {
         match &self.end_eval {
-            Some(e) if self.params == self.validated && same_inputs(&e.inputs, &self.inputs) => {
+            Some(e)
+                if self.params.same_bits(&self.validated)
+                    && same_inputs(&e.inputs, &self.inputs) =>
+            {
                 let mut out = e.out;
                 out.validity = Limits::of(&self.params).check(&Sample::of(&out, self.inputs.vx));
                 out
@@ -477,7 +480,7 @@ impl Model {
         if !(h.is_finite() && h > 0.0) {
             return Err(StepError::InvalidStepSize(h));
         }
-        let params_same = self.params == self.validated;
+        let params_same = self.params.same_bits(&self.validated);
         if !params_same {
             self.params.validate().map_err(StepError::Param)?;
         }

@@ -119,6 +119,124 @@ pub struct Params {
     pub max_step: f64,
 }
 
+impl Params {
+    /// Whether every parameter has the same bits as in `other`: the model's check that nothing
+    /// changed since the last validation, made at every step and every read after one. The
+    /// derived `==` compares field by field with a branch each; this folds them without one
+    /// (a 0.0 that became -0.0 counts as a change, and a NaN never passes validation).
+    #[inline]
+    pub fn same_bits(&self, other: &Params) -> bool {
+        // Destructured, so that a new parameter cannot be left out.
+        let Params {
+            mass,
+            izz,
+            l_nw,
+            l_mw,
+            cs_nw,
+            cs_mw,
+            bulk_modulus,
+            actuator_volume,
+            piston_area,
+            pinion_radius,
+            damping,
+            load_stiffness,
+            inertia,
+            caster_length,
+            sas_nw,
+            nose_wheels,
+            system_pressure,
+            handwheel_limit,
+            pedal_limit,
+            vx_min,
+            max_steer_rate,
+            cmd_bandwidth,
+            kp,
+            ki,
+            kd,
+            castor_damping,
+            limit_torque,
+            max_internal_step,
+            tyre_model,
+            mu,
+            mf_shape,
+            mf_curvature,
+            scrub_model,
+            wheel_spacing,
+            contact_patch_radius,
+            twist_relaxation_length,
+            supply_flow_limit,
+            hydraulic_model,
+            on_invalid,
+            return_pressure,
+            valve_rated_flow,
+            valve_rated_pressure_drop,
+            pressure_gain,
+            leakage_coefficient,
+            relief_pressure,
+            relief_conductance,
+            linear_slip_limit,
+            integrator,
+            rel_tol,
+            abs_tol,
+            min_step,
+            max_step,
+        } = self;
+        let diff = (mass.to_bits() ^ other.mass.to_bits())
+            | (izz.to_bits() ^ other.izz.to_bits())
+            | (l_nw.to_bits() ^ other.l_nw.to_bits())
+            | (l_mw.to_bits() ^ other.l_mw.to_bits())
+            | (cs_nw.to_bits() ^ other.cs_nw.to_bits())
+            | (cs_mw.to_bits() ^ other.cs_mw.to_bits())
+            | (bulk_modulus.to_bits() ^ other.bulk_modulus.to_bits())
+            | (actuator_volume.to_bits() ^ other.actuator_volume.to_bits())
+            | (piston_area.to_bits() ^ other.piston_area.to_bits())
+            | (pinion_radius.to_bits() ^ other.pinion_radius.to_bits())
+            | (damping.to_bits() ^ other.damping.to_bits())
+            | (load_stiffness.to_bits() ^ other.load_stiffness.to_bits())
+            | (inertia.to_bits() ^ other.inertia.to_bits())
+            | (caster_length.to_bits() ^ other.caster_length.to_bits())
+            | (sas_nw.to_bits() ^ other.sas_nw.to_bits())
+            | u64::from((nose_wheels ^ other.nose_wheels).unsigned_abs())
+            | (system_pressure.to_bits() ^ other.system_pressure.to_bits())
+            | (handwheel_limit.to_bits() ^ other.handwheel_limit.to_bits())
+            | (pedal_limit.to_bits() ^ other.pedal_limit.to_bits())
+            | (vx_min.to_bits() ^ other.vx_min.to_bits())
+            | (max_steer_rate.to_bits() ^ other.max_steer_rate.to_bits())
+            | (cmd_bandwidth.to_bits() ^ other.cmd_bandwidth.to_bits())
+            | (kp.to_bits() ^ other.kp.to_bits())
+            | (ki.to_bits() ^ other.ki.to_bits())
+            | (kd.to_bits() ^ other.kd.to_bits())
+            | (castor_damping.to_bits() ^ other.castor_damping.to_bits())
+            | u64::from(limit_torque ^ other.limit_torque)
+            | (max_internal_step.to_bits() ^ other.max_internal_step.to_bits())
+            | u64::from((tyre_model ^ other.tyre_model).unsigned_abs())
+            | (mu.to_bits() ^ other.mu.to_bits())
+            | (mf_shape.to_bits() ^ other.mf_shape.to_bits())
+            | (mf_curvature.to_bits() ^ other.mf_curvature.to_bits())
+            | u64::from((scrub_model ^ other.scrub_model).unsigned_abs())
+            | (wheel_spacing.to_bits() ^ other.wheel_spacing.to_bits())
+            | (contact_patch_radius.to_bits() ^ other.contact_patch_radius.to_bits())
+            | (twist_relaxation_length.to_bits() ^ other.twist_relaxation_length.to_bits())
+            | (supply_flow_limit.to_bits() ^ other.supply_flow_limit.to_bits())
+            | u64::from((hydraulic_model ^ other.hydraulic_model).unsigned_abs())
+            | u64::from((on_invalid ^ other.on_invalid).unsigned_abs())
+            | (return_pressure.to_bits() ^ other.return_pressure.to_bits())
+            | (valve_rated_flow.to_bits() ^ other.valve_rated_flow.to_bits())
+            | (valve_rated_pressure_drop.to_bits() ^ other.valve_rated_pressure_drop.to_bits())
+            | (pressure_gain.to_bits() ^ other.pressure_gain.to_bits())
+            | (leakage_coefficient.to_bits() ^ other.leakage_coefficient.to_bits())
+            | (relief_pressure.to_bits() ^ other.relief_pressure.to_bits())
+            | (relief_conductance.to_bits() ^ other.relief_conductance.to_bits())
+            | (linear_slip_limit.to_bits() ^ other.linear_slip_limit.to_bits())
+            | u64::from((integrator ^ other.integrator).unsigned_abs())
+            | (rel_tol.to_bits() ^ other.rel_tol.to_bits())
+            | (abs_tol.to_bits() ^ other.abs_tol.to_bits())
+            | (min_step.to_bits() ^ other.min_step.to_bits())
+            | (max_step.to_bits() ^ other.max_step.to_bits());
+        diff == 0
+    }
+}
+
 /// A parameter value the model refuses, with the parameter's name and the reason.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ParamError {

@@ -73,11 +73,15 @@ static CAPABILITIES: Capabilities = Capabilities {
     provides_directional_derivative: false,
 };
 
+/// Where each value reference is among [`VARIABLES`], for the FMI getters and setters.
+static VR_INDEX: [u16; fmi_interface::vr_index_len(VARIABLES)] = fmi_interface::vr_index(VARIABLES);
+
 static INTERFACE: Interface<'static, Lag> = Interface {
     model_name: "Lag",
     description: "first-order lag",
     version: "1.0",
     variables: VARIABLES,
+    vr_index: &VR_INDEX,
     units: &[fmi_interface::units::SECOND],
     capabilities: &CAPABILITIES,
     model_exchange: None,

@@ -344,12 +344,16 @@ pub static LOG_CATEGORIES: &[(&str, &str)] = &[
 /// The default experiment: start time, stop time and communication step size (s).
 pub const DEFAULT_EXPERIMENT: (f64, f64, f64) = (0.0, 20.0, 1e-3);
 
+/// Where each value reference is among [`VARIABLES`], for the FMI getters and setters.
+static VR_INDEX: [u16; fmi_interface::vr_index_len(VARIABLES)] = fmi_interface::vr_index(VARIABLES);
+
 /// The interface of this build.
 pub static INTERFACE: Interface<'static, Steering> = Interface {
     model_name: MODEL_NAME,
     description: DESCRIPTION,
     version: fmi_interface::VERSION,
     variables: VARIABLES,
+    vr_index: &VR_INDEX,
     units: UNITS,
     capabilities: &CAPABILITIES,
     model_exchange: Some(&MODEL_EXCHANGE),
