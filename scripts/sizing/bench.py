@@ -5,16 +5,25 @@ Usage (after scripts/size has built the FMU and nws-case, or with $NWS_FMU and $
 
     PYTHONPATH=scripts .venv/bin/python -m sizing.bench [--cases 200] [--stop-time 20] [--integrator 0|1]
 
+For instruction counts, which are repeatable on a loaded machine, `--write-lines FILE` writes
+the case lines instead of running them (the bench's cases, or with `--case-file TOML --every N`
+every N-th validated case of a case file), to feed nws-case under callgrind:
+
+    PYTHONPATH=scripts .venv/bin/python -m sizing.bench --case-file scripts/cases/default.toml \
+        --every 10 --integrator 1 --write-lines /tmp/lines.jsonl
+    valgrind --tool=callgrind target/release/nws-case --fmu build/NoseWheelSteering.fmu < /tmp/lines.jsonl
+
 Every case is a hand-wheel step (5°–70°) at 0–4 m/s, `--stop-time` s at 1 ms steps, the
 default matrix's typical case, with the FMU's `integrator` (0 fixed-substep RK4, 1 the
 error-controlled one, the default) unless `--integrator` sets it. Prints one line per way of
 running; the results of the three runs are checked to be identical, and every case must run
 to its end.
 
-nws-case stops a case at the first fmi2Warning, and these cases leave the model's validity
-range (the transient needs more than the supply pressure, the steady turn takes the linear
-tyre past its slip limit: docs/model.md §7), which the FMU reports as a warning. So that they
-run to the end, the benchmark raises the validity limits: `linear_slip_limit` to 1e9 rad and,
+These cases leave the model's validity range (the transient needs more than the supply
+pressure, the steady turn takes the linear tyre past its slip limit: docs/model.md §7), which
+the FMU reports as a warning. nws-case runs a case to its end whatever its flags say (it
+reports them); an earlier version stopped at the first warning, and so that the figures stay
+comparable with the ones measured then, the benchmark raises the validity limits: `linear_slip_limit` to 1e9 rad and,
 in the cases without `limit_torque`, `system_pressure` (and `relief_pressure`, which must not
 be below it) to 1e9 Pa. Neither enters the paper's equations other than through the flags,
 `required_piston_area` and, with `limit_torque`, the torque limit, which those cases keep:
@@ -55,6 +64,25 @@ def make_cases(n: int, stop_time: float, integrator: int | None = None) -> list[
     return lines
 
 
+def case_file_lines(a) -> list[str]:
+    """Every `a.every`-th validated case of `a.case_file`, with `integrator` set if asked."""
+    import json
+    from pathlib import Path
+
+    from sizing import cli
+    from sizing.fmu import read_model
+
+    model = read_model(a.nws_case, a.fmu)
+    cases = cli.validated(Path(a.case_file), Path(a.nws_case), Path(a.fmu), model)
+    lines = []
+    for c in cases[:: max(1, a.every)]:
+        case = json.loads(runner.case_line(c.json))
+        if a.integrator is not None:
+            case.setdefault("parameters", {})["integrator"] = a.integrator
+        lines.append(runner.case_line(case))
+    return lines
+
+
 def child_cpu() -> float:
     r = resource.getrusage(resource.RUSAGE_CHILDREN)
     return r.ru_utime + r.ru_stime
@@ -77,7 +105,16 @@ def main(argv=None) -> int:
                    help="the FMU's integrator parameter (default: the FMU's default)")
     p.add_argument("--fmu", default=str(default_fmu()))
     p.add_argument("--nws-case", default=str(default_exe()))
+    p.add_argument("--write-lines", metavar="FILE", help="write the case lines to FILE and run nothing")
+    p.add_argument("--case-file", metavar="TOML", help="with --write-lines: the cases of a case file")
+    p.add_argument("--every", type=int, default=1, help="with --case-file: every N-th case, sorted by id")
     a = p.parse_args(argv)
+    if a.write_lines:
+        lines = (case_file_lines(a) if a.case_file else make_cases(a.cases, a.stop_time, a.integrator))
+        with open(a.write_lines, "w") as f:
+            f.writelines(line + "\n" for line in lines)
+        print(f"wrote {len(lines)} case lines to {a.write_lines}")
+        return 0
     lines = make_cases(a.cases, a.stop_time, a.integrator)
     steps = round(a.stop_time / 1e-3)
     ids = [runner.batch_ids([x])[0] for x in lines]
