@@ -54,6 +54,14 @@ pub const RETRY: u32 = 64;
 /// step with `limit_torque`), far less than a sliding mode would.
 pub const BUDGET: u32 = 4;
 
+/// Where the fixed substeps cannot be used (free castor, or unstable there), the
+/// error-controlled method may spend up to this many times what the default 0.1 ms fixed
+/// substeps would cost for the whole step (about 41 000 evaluations, some 40 ms, for 1 ms):
+/// far more than any parameter set within reach needs (a 1 000 cm² piston in castor takes at
+/// most about 24 times), and a bound on what an absurdly stiff one can cost before the step is
+/// refused.
+pub const STIFF_BUDGET: u32 = 1_000;
+
 /// A fallback substep whose state moved by more than this fraction of its scale (the state's
 /// nominal plus its size) away from the trapezoid of its end slopes is no approximation of the
 /// solution but the fixed method's instability: a mode too stiff for the substep.
@@ -177,6 +185,12 @@ pub(crate) fn advance<O: Observer, const K: u8>(
     let fixed_cost =
         4 * integrator::substeps(h, p.max_internal_step).min(u64::from(u32::MAX / 32)) as u32 + 1;
     let mut budget = BUDGET * fixed_cost;
+    // Set where the fixed substeps cannot be used: the budget is then STIFF_BUDGET's.
+    let mut stiff = false;
+    let default_substeps = integrator::substeps(h, Params::DEFAULT.max_internal_step);
+    let stiff_budget = (4 * default_substeps.min(u64::from(u32::MAX)) + 1)
+        .saturating_mul(u64::from(STIFF_BUDGET))
+        .min(u64::from(u32::MAX / 2)) as u32;
     if ctrl.h.is_nan() || ctrl.h <= 0.0 {
         ctrl.h = p.max_internal_step;
     }
@@ -185,7 +199,7 @@ pub(crate) fn advance<O: Observer, const K: u8>(
         // bypass stiffens as (A r)²: past about 250 cm² the fixed substeps are unstable there
         // (docs/model.md §8.2). The error-controlled method takes the whole step.
         ctrl.skip = 0;
-        budget = u32::MAX;
+        (stiff, budget) = (true, stiff_budget);
     }
     if ctrl.skip > 0 {
         ctrl.skip -= 1;
@@ -193,7 +207,7 @@ pub(crate) fn advance<O: Observer, const K: u8>(
             Some(end) => return Ok(end),
             None => {
                 ctrl.skip = 0;
-                budget = u32::MAX;
+                (stiff, budget) = (true, stiff_budget);
             }
         }
     }
@@ -203,14 +217,21 @@ pub(crate) fn advance<O: Observer, const K: u8>(
     let mut last_err = f64::NAN;
     while t < h {
         if w.stats.evaluations > budget {
+            if stiff {
+                return Err(StepError::TooStiff {
+                    time: w.t0 + t,
+                    h,
+                    evaluations: w.stats.evaluations,
+                });
+            }
             match guarded_fallback(f, p, t, h, x, k1, out, w) {
                 Some(end) => {
                     ctrl.skip = RETRY - 1;
                     return Ok(end);
                 }
                 // The fixed substeps are unstable here (a mode stiffer than they can take):
-                // the error-controlled method goes on, at whatever it costs.
-                None => budget = u32::MAX,
+                // the error-controlled method goes on, within STIFF_BUDGET.
+                None => (stiff, budget) = (true, stiff_budget),
             }
         }
         let remaining = h - t;

@@ -29,6 +29,7 @@ pub mod scalar;
 pub mod sensitivity;
 pub mod sizing;
 pub mod state;
+pub mod step_error;
 pub mod tyre;
 pub mod validity;
 pub mod valve;

@@ -2,7 +2,7 @@
 
 mod common;
 use common::*;
-use fmu_core::{Model, Params, StepError};
+use fmu_core::{Model, Params, SteeringMode, StepError};
 
 fn refused(set: impl Fn(&mut Params), name: &str) {
     let mut p = Params::DEFAULT;
@@ -226,4 +226,54 @@ fn valve_model_defaults_are_the_documented_ones() {
     assert_eq!(p.relief_conductance, 1e-10);
     assert!((p.linear_slip_limit - 0.0872665).abs() < 1e-7);
     valve(p).validate().unwrap();
+}
+
+#[test]
+fn a_far_too_stiff_step_is_refused_after_a_bounded_effort() {
+    // The valve model in free castor with a 1 m² piston: the bypass's time constant
+    // C castor_damping / (A r)² is 1e4 times shorter than at the 1 000 cm² top of the sizing
+    // bracket (about 26 ns), so the error-controlled steps, which follow it, would need some
+    // 70 000 evaluations per 1 ms. The step is refused as too stiff after STIFF_BUDGET times
+    // the cost of the default fixed substeps, and the model is left as it was.
+    let p = valve(Params {
+        piston_area: 1.0,
+        ..Params::DEFAULT
+    });
+    let mut m = model_with(p);
+    m.inputs.steering_mode = SteeringMode::Off;
+    let mut x = *m.state();
+    x[fmu_core::state::DELTA] = 0.2;
+    m.set_state(x).unwrap();
+    let before = m.clone();
+    match m.do_step(1e-3) {
+        Err(e @ StepError::TooStiff { evaluations, .. }) => {
+            let cap = fmu_core::adaptive::STIFF_BUDGET * 41;
+            assert!(
+                evaluations > cap && evaluations < cap + 100,
+                "{evaluations}"
+            );
+            let text = e.to_string();
+            assert!(
+                text.contains("stiffer") && text.contains("not taken"),
+                "{text}"
+            );
+        }
+        other => panic!("{other:?}"),
+    }
+    assert_eq!(m, before);
+    // A 1 000 cm² piston, the top of the sizing bracket, takes the same castor step.
+    let mut m = model_with(valve(Params {
+        piston_area: 0.1,
+        ..Params::DEFAULT
+    }));
+    m.inputs.steering_mode = SteeringMode::Off;
+    m.set_state(x).unwrap();
+    let mut most = 0;
+    for _ in 0..100 {
+        m.do_step(1e-3).unwrap();
+        most = most.max(m.last_step_stats().evaluations);
+    }
+    assert!(m.outputs().first_non_finite().is_none());
+    // Far below the budget (measured: at most 990, in the first step).
+    assert!((300..2_000).contains(&most), "{most} evaluations in a step");
 }

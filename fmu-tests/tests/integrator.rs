@@ -140,6 +140,46 @@ fn a_step_that_cannot_meet_the_tolerance_above_min_step_is_discarded_with_a_mess
 }
 
 #[test]
+fn a_far_too_stiff_castor_step_is_discarded_with_a_message() {
+    // The valve model with a 1 m² piston: the castor bypass's time constant is some 26 ns, and
+    // integrator 1, which cannot hand such a step over to the fixed substeps, refuses it after
+    // its budget (docs/model.md §8.2) instead of running for minutes.
+    let fmu = fmu();
+    let inst = configuring(&fmu);
+    assert_eq!(
+        inst.set_integer(fmu.vr("hydraulic_model"), 1),
+        fmi2Status::OK
+    );
+    assert_eq!(inst.set_real(fmu.vr("piston_area"), 1.0), fmi2Status::OK);
+    assert_eq!(
+        inst.set_real(fmu.vr("handwheel_cmd"), 10.0 * DEG),
+        fmi2Status::OK
+    );
+    exit_init(&inst);
+    let mut t = 0.0;
+    let mut discarded = None;
+    for k in 0..2000 {
+        if k == 1000 {
+            assert_eq!(inst.set_integer(fmu.vr("steering_mode"), 0), fmi2Status::OK);
+        }
+        match inst.do_step(t, 1e-3) {
+            fmi2Status::OK | fmi2Status::Warning => t = (k + 1) as f64 * 1e-3,
+            fmi2Status::Discard => {
+                discarded = Some(k);
+                break;
+            }
+            s => panic!("step {k}: {s:?} {}", last_message(&inst)),
+        }
+    }
+    let k = discarded.expect("a discarded step");
+    assert!(k >= 1000, "discarded at step {k}, before free castor");
+    let msg = last_message(&inst);
+    for part in ["integrator 1", "stiffer", "piston_area", "not taken"] {
+        assert!(msg.contains(part), "{msg}");
+    }
+}
+
+#[test]
 fn both_integrators_agree_on_the_default_experiment() {
     let fmu = fmu();
     let run = |integrator: i32| {

@@ -207,6 +207,7 @@ impl FmuModel for Nws {
                 e @ (StepError::NonFiniteState(_)
                 | StepError::NonFiniteOutput(_)
                 | StepError::ToleranceNotMet { .. }
+                | StepError::TooStiff { .. }
                 | StepError::Invalid {
                     policy: OnInvalid::Discard,
                     ..
