@@ -7,29 +7,9 @@ mod common;
 
 use std::ptr::null_mut;
 
-use common::{deserialize, get_integer, get_state, serialize, set_state};
+use common::{deserialize, from_hex, get_integer, get_state, json_list, serialize, set_state};
 use fmi_sys::*;
 use fmu_tests::{default_fmu_path, Fmu};
-
-/// `f64::from_bits` of a hex-float text as Python's `float.hex()` writes it.
-fn from_hex(s: &str) -> f64 {
-    let neg = s.starts_with('-');
-    let s = s.trim_start_matches('-').trim_start_matches("0x");
-    let (mantissa, exp) = s.split_once('p').unwrap();
-    let (int, frac) = mantissa.split_once('.').unwrap_or((mantissa, ""));
-    let mut m = u64::from_str_radix(int, 16).unwrap() as f64;
-    let mut scale = 1.0 / 16.0;
-    for c in frac.chars() {
-        m += c.to_digit(16).unwrap() as f64 * scale;
-        scale /= 16.0;
-    }
-    let x = m * 2f64.powi(exp.parse().unwrap());
-    if neg {
-        -x
-    } else {
-        x
-    }
-}
 
 #[test]
 fn a_state_serialized_by_the_format_2_binary_continues_bit_for_bit_with_integrator_0() {
@@ -37,15 +17,7 @@ fn a_state_serialized_by_the_format_2_binary_continues_bit_for_bit_with_integrat
     let bytes = std::fs::read(format!("{dir}/state_v2.bin")).unwrap();
     assert_eq!(u32::from_le_bytes(bytes[8..12].try_into().unwrap()), 2);
     let json = std::fs::read_to_string(format!("{dir}/state_v2.json")).unwrap();
-    let list = |key: &str| -> Vec<String> {
-        let at = json.find(&format!("\"{key}\": [")).unwrap();
-        let body = &json[at..];
-        let body = &body[body.find('[').unwrap() + 1..body.find(']').unwrap()];
-        body.split(',')
-            .map(|s| s.trim().trim_matches('"').to_string())
-            .filter(|s| !s.is_empty())
-            .collect()
-    };
+    let list = |key: &str| json_list(&json, key);
     let (names, at, later) = (list("outputs"), list("at"), list("later"));
     assert_eq!((names.len(), at.len(), later.len()), (24, 24, 24));
     let fmu = Fmu::load(&default_fmu_path()).unwrap_or_else(|e| panic!("{e}"));

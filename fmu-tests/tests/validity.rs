@@ -7,7 +7,10 @@ mod common;
 
 use std::ptr::null_mut;
 
-use common::{deserialize, exit_init, get_state, last_successful_time, serialize, set_state};
+use common::{
+    deserialize, exit_init, from_hex, get_state, json_list, last_successful_time, serialize,
+    set_state,
+};
 use fmi_sys::*;
 use fmu_tests::{default_fmu_path, Fmu, Instance, LogRecord};
 
@@ -370,26 +373,6 @@ fn a_valve_model_state_round_trips_through_its_bytes_bit_for_bit() {
     );
 }
 
-/// `f64::from_bits` of a hex-float text written by Python's `float.hex()`.
-fn from_hex(s: &str) -> f64 {
-    let neg = s.starts_with('-');
-    let s = s.trim_start_matches('-').trim_start_matches("0x");
-    let (mantissa, exp) = s.split_once('p').unwrap();
-    let (int, frac) = mantissa.split_once('.').unwrap_or((mantissa, ""));
-    let mut m = u64::from_str_radix(int, 16).unwrap() as f64;
-    let mut scale = 1.0 / 16.0;
-    for c in frac.chars() {
-        m += c.to_digit(16).unwrap() as f64 * scale;
-        scale /= 16.0;
-    }
-    let x = m * 2f64.powi(exp.parse().unwrap());
-    if neg {
-        -x
-    } else {
-        x
-    }
-}
-
 #[test]
 fn a_state_serialized_by_the_format_1_binary_is_still_read() {
     // tests/data/state_v1.{bin,json}: bytes written by the binary of commit 89725de (the last
@@ -398,15 +381,7 @@ fn a_state_serialized_by_the_format_1_binary_is_still_read() {
     let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data");
     let bytes = std::fs::read(format!("{dir}/state_v1.bin")).unwrap();
     let json = std::fs::read_to_string(format!("{dir}/state_v1.json")).unwrap();
-    let list = |key: &str| -> Vec<String> {
-        let at = json.find(&format!("\"{key}\": [")).unwrap();
-        let body = &json[at..];
-        let body = &body[body.find('[').unwrap() + 1..body.find(']').unwrap()];
-        body.split(',')
-            .map(|s| s.trim().trim_matches('"').to_string())
-            .filter(|s| !s.is_empty())
-            .collect()
-    };
+    let list = |key: &str| json_list(&json, key);
     let (names, at, later) = (list("outputs"), list("at"), list("later"));
     let fmu = fmu();
     let inst = configured(&fmu, &[], &[]);

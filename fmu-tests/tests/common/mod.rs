@@ -365,3 +365,35 @@ pub fn deserialize(fmu: &Fmu, inst: &Instance, bytes: &[u8], s: &mut fmi2FMUstat
     // SAFETY: `bytes` has `bytes.len()` elements; `s` is a valid out-pointer.
     unsafe { (fmu.f.fmi2DeSerializeFMUstate)(inst.c, bytes.as_ptr().cast(), bytes.len(), s) }
 }
+
+/// `f64::from_bits` of a hex-float text as Python's `float.hex()` writes it (the recorded
+/// outputs of `tests/data/state_v*.json`).
+pub fn from_hex(s: &str) -> f64 {
+    let neg = s.starts_with('-');
+    let s = s.trim_start_matches('-').trim_start_matches("0x");
+    let (mantissa, exp) = s.split_once('p').unwrap();
+    let (int, frac) = mantissa.split_once('.').unwrap_or((mantissa, ""));
+    let mut m = u64::from_str_radix(int, 16).unwrap() as f64;
+    let mut scale = 1.0 / 16.0;
+    for c in frac.chars() {
+        m += c.to_digit(16).unwrap() as f64 * scale;
+        scale /= 16.0;
+    }
+    let x = m * 2f64.powi(exp.parse().unwrap());
+    if neg {
+        -x
+    } else {
+        x
+    }
+}
+
+/// The strings of the flat list `"key": [...]` in the small JSON files of `tests/data`.
+pub fn json_list(json: &str, key: &str) -> Vec<String> {
+    let at = json.find(&format!("\"{key}\": [")).unwrap();
+    let body = &json[at..];
+    let body = &body[body.find('[').unwrap() + 1..body.find(']').unwrap()];
+    body.split(',')
+        .map(|s| s.trim().trim_matches('"').to_string())
+        .filter(|s| !s.is_empty())
+        .collect()
+}
