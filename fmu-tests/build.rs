@@ -2,11 +2,9 @@
 
 fn main() {
     println!("cargo:rerun-if-changed=build.rs");
-    println!("cargo:rerun-if-changed=c/logger.c");
     println!("cargo:rerun-if-changed=c/layout.c");
     println!("cargo:rerun-if-changed=c/layout3.c");
     cc::Build::new()
-        .file("c/logger.c")
         .file("c/layout.c")
         .file("c/layout3.c")
         .std("c11")

@@ -1,8 +1,8 @@
 //! Test importer for the NoseWheelSteering FMU: unpacks the `.fmu`, loads the shared library
 //! with `libloading` and drives it through the FMI 2.0 C API, as a co-simulation master does.
 //!
-//! The variadic FMI logger is written in C (`c/logger.c`); it formats each message and hands
-//! the text to [`nws_test_log_sink`], which records it in the instance's [`LogSink`]. The FMI 3.0
+//! The variadic FMI logger is the project's C one (`fmi2-logger`); it formats each message and
+//! hands the text to [`log_sink`], which records it in the instance's [`LogSink`]. The FMI 3.0
 //! importer is [`fmi3`].
 
 use std::ffi::{c_char, c_int, c_void, CStr, CString};
@@ -28,10 +28,22 @@ pub struct LogRecord {
 }
 
 /// The importer's component environment: collects the messages of one instance.
-#[derive(Debug, Default)]
+#[repr(C)]
+#[derive(Debug)]
 pub struct LogSink {
+    /// Where the C logger sends the messages: [`log_sink`] (first, as `fmi2-logger` needs).
+    target: fmi2_logger::Target,
     /// Every message received, in order.
     pub records: Mutex<Vec<LogRecord>>,
+}
+
+impl Default for LogSink {
+    fn default() -> Self {
+        LogSink {
+            target: fmi2_logger::Target { sink: log_sink },
+            records: Mutex::default(),
+        }
+    }
 }
 
 impl LogSink {
@@ -56,10 +68,9 @@ fn c_text(p: *const c_char) -> String {
     unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned()
 }
 
-/// Receives every FMU log message after `c/logger.c` has formatted its printf arguments.
+/// Receives every FMU log message after the C logger has formatted its printf arguments.
 /// `component_environment` must be a `*const LogSink` (or NULL, then the message is dropped).
-#[no_mangle]
-pub extern "C" fn nws_test_log_sink(
+pub extern "C" fn log_sink(
     component_environment: *mut c_void,
     instance_name: *const c_char,
     status: c_int,
@@ -82,18 +93,9 @@ pub extern "C" fn nws_test_log_sink(
     }
 }
 
-extern "C" {
-    fn nws_test_logger_ptr() -> *mut c_void;
-}
-
 /// The C logger as an `fmi2CallbackLogger`.
 pub fn c_logger() -> fmi2CallbackLogger {
-    // SAFETY: returns the address of `nws_test_logger`, a C function whose signature is the
-    // FMI logger's with `int` for the `fmi2Status` enum (same ABI as the transparent newtype).
-    unsafe {
-        let p = nws_test_logger_ptr();
-        std::mem::transmute::<*mut c_void, fmi2CallbackLogger>(p)
-    }
+    fmi2_logger::logger()
 }
 
 /// Resolves one symbol into a typed function pointer.

@@ -2,10 +2,10 @@
 //! `$TMPDIR`, its `binaries/linux64/<modelIdentifier>.so` loaded with `libloading`, and the
 //! FMI 2.0 Co-Simulation functions the runner calls, as typed function pointers.
 //!
-//! The variadic FMI logger is C (`c/logger.c`); it formats each message and hands the text to
-//! [`nws_case_log_sink`], which keeps it in the instance's [`Messages`].
+//! The variadic FMI logger is the project's C one (`fmi2-logger`); it formats each message and
+//! hands the text to [`log_sink`], which keeps it in the instance's [`Messages`].
 
-use std::ffi::{c_char, c_void, CStr, CString};
+use std::ffi::{c_char, c_int, c_void, CStr, CString};
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 
@@ -13,14 +13,28 @@ use fmi_sys::*;
 
 use crate::model_description::{self, ModelDescription};
 
-/// The messages one instance logged since they were last taken.
-#[derive(Debug, Default)]
-pub struct Messages(Mutex<Vec<String>>);
+/// The messages one instance logged since they were last taken: its component environment.
+#[repr(C)]
+#[derive(Debug)]
+pub struct Messages {
+    /// Where the C logger sends them: [`log_sink`] (first, as `fmi2-logger` needs).
+    target: fmi2_logger::Target,
+    list: Mutex<Vec<String>>,
+}
+
+impl Default for Messages {
+    fn default() -> Self {
+        Messages {
+            target: fmi2_logger::Target { sink: log_sink },
+            list: Mutex::default(),
+        }
+    }
+}
 
 impl Messages {
     /// The messages so far, joined with "; " ("no message" when there is none), and forgets them.
     pub fn take(&self) -> String {
-        let m = match self.0.lock() {
+        let m = match self.list.lock() {
             Ok(mut m) => std::mem::take(&mut *m),
             Err(_) => Vec::new(),
         };
@@ -32,10 +46,16 @@ impl Messages {
     }
 }
 
-/// Receives every FMU log message after `c/logger.c` has formatted it.
-/// `component_environment` is the `*const Messages` of the instance (NULL: dropped).
-#[no_mangle]
-pub extern "C" fn nws_case_log_sink(component_environment: *mut c_void, formatted: *const c_char) {
+/// Receives every FMU log message after the C logger has formatted it (the instance name,
+/// status and category are not kept). `component_environment` is the `*const Messages` of the
+/// instance (NULL: dropped).
+extern "C" fn log_sink(
+    component_environment: *mut c_void,
+    _instance_name: *const c_char,
+    _status: c_int,
+    _category: *const c_char,
+    formatted: *const c_char,
+) {
     if component_environment.is_null() || formatted.is_null() {
         return;
     }
@@ -45,19 +65,9 @@ pub extern "C" fn nws_case_log_sink(component_environment: *mut c_void, formatte
         .into_owned();
     // SAFETY: every instance is created with a pointer to its live, boxed `Messages`.
     let messages = unsafe { &*component_environment.cast::<Messages>() };
-    if let Ok(mut m) = messages.0.lock() {
+    if let Ok(mut m) = messages.list.lock() {
         m.push(text);
     }
-}
-
-extern "C" {
-    fn nws_case_logger_ptr() -> *mut c_void;
-}
-
-fn c_logger() -> fmi2CallbackLogger {
-    // SAFETY: the address of `nws_case_logger`, a C function with the FMI logger's signature
-    // (`int` for the `fmi2Status` enum: the same ABI as the transparent newtype).
-    unsafe { std::mem::transmute::<*mut c_void, fmi2CallbackLogger>(nws_case_logger_ptr()) }
 }
 
 /// Resolves one symbol into a typed function pointer.
@@ -159,7 +169,7 @@ impl Fmu {
     pub fn instantiate(&self, name: &str) -> Result<Instance<'_>, String> {
         let messages = Box::new(Messages::default());
         let callbacks = fmi2CallbackFunctions {
-            logger: c_logger(),
+            logger: fmi2_logger::logger(),
             allocateMemory: None,
             freeMemory: None,
             stepFinished: None,

@@ -1,4 +1,4 @@
-//! Compiles the C half of the runner's FMI logger (`c/logger.c`) into `nws_case_c`.
+//! Compiles the C logger (`c/logger.c`) into `fmi2_logger_c`.
 
 fn main() {
     println!("cargo:rerun-if-changed=build.rs");
@@ -8,5 +8,5 @@ fn main() {
         .std("c11")
         .warnings(true)
         .extra_warnings(true)
-        .compile("nws_case_c");
+        .compile("fmi2_logger_c");
 }
