@@ -164,17 +164,17 @@ const FINALS: [(&str, &str); 11] = [
 pub struct Probe {
     /// steer_angle_ref, steer_angle, steer_rate, flow_rate, slip_angle_nose, supply_flow
     track: [fmi2ValueReference; 6],
-    /// `castor_active`, when the FMU has it: flow in free castor is not pump flow.
-    castor: Option<fmi2ValueReference>,
     /// handwheel_limit, pedal_limit: the authority limits of the pilot's command.
     limits: [fmi2ValueReference; 2],
     /// Indices of handwheel_cmd, pedal_cmd, steering_mode and fault among the variables.
     command: [usize; 4],
-    booleans: Vec<(String, fmi2ValueReference)>,
-    /// The value references of `booleans`, read in one call.
+    /// The names of the Boolean outputs and, in the same order, their value references (read
+    /// in one call).
+    boolean_names: Vec<String>,
     boolean_vrs: Vec<fmi2ValueReference>,
-    /// Where `castor_active` is among `booleans`.
-    castor_index: Option<usize>,
+    /// Where `castor_active` is among them, when the FMU has it: flow in free castor is not
+    /// pump flow.
+    castor: Option<usize>,
     finals: Vec<(&'static str, fmi2ValueReference)>,
     /// The time series columns: every input and output.
     series: Vec<Var>,
@@ -183,11 +183,10 @@ pub struct Probe {
 impl Probe {
     pub fn new(md: &ModelDescription) -> Result<Probe, String> {
         let vr = |n: &str| md.get(n).map(|v| v.vr);
-        let booleans: Vec<(String, fmi2ValueReference)> = md
+        let booleans: Vec<&Var> = md
             .vars
             .iter()
             .filter(|v| v.causality == "output" && v.ty == Ty::Boolean)
-            .map(|v| (v.name.clone(), v.vr))
             .collect();
         Ok(Probe {
             track: [
@@ -198,7 +197,6 @@ impl Probe {
                 vr("slip_angle_nose")?,
                 vr("supply_flow")?,
             ],
-            castor: vr("castor_active").ok(),
             limits: [vr("handwheel_limit")?, vr("pedal_limit")?],
             command: [
                 index(md, "handwheel_cmd")?,
@@ -206,9 +204,9 @@ impl Probe {
                 index(md, "steering_mode")?,
                 index(md, "fault")?,
             ],
-            booleans: booleans.clone(),
-            boolean_vrs: booleans.iter().map(|(_, vr)| *vr).collect(),
-            castor_index: booleans.iter().position(|(n, _)| n == "castor_active"),
+            boolean_names: booleans.iter().map(|v| v.name.clone()).collect(),
+            boolean_vrs: booleans.iter().map(|v| v.vr).collect(),
+            castor: booleans.iter().position(|v| v.name == "castor_active"),
             finals: FINALS
                 .iter()
                 .map(|(key, var)| Ok((*key, vr(var)?)))
@@ -274,7 +272,7 @@ impl Stats {
     fn flow(&mut self, inst: &Instance, probe: &Probe) -> Result<(), String> {
         let q = read_real(inst, probe.track[3])?;
         let engaged = match probe.castor {
-            Some(vr) => !read_bool(inst, vr)?,
+            Some(i) => !read_bool(inst, probe.boolean_vrs[i])?,
             None => true,
         };
         if engaged {
@@ -301,7 +299,7 @@ impl Stats {
             *e |= b;
             *a &= b;
         }
-        let castor = probe.castor_index.is_some_and(|i| self.now[i] != fmi2False);
+        let castor = probe.castor.is_some_and(|i| self.now[i] != fmi2False);
         if settled {
             self.settled_supply_flow = self.settled_supply_flow.max(v[5]);
         }
@@ -357,9 +355,9 @@ pub fn simulate(
         max_slip: 0.0,
         peak_flow_engaged: 0.0,
         settled_supply_flow: 0.0,
-        ever: vec![false; probe.booleans.len()],
-        always: vec![true; probe.booleans.len()],
-        now: vec![fmi2False; probe.booleans.len()],
+        ever: vec![false; probe.boolean_vrs.len()],
+        always: vec![true; probe.boolean_vrs.len()],
+        now: vec![fmi2False; probe.boolean_vrs.len()],
     };
     // The ramps the FMU interpolates itself (its continuous Real inputs, when it can), with
     // the rate last given: a ramp fed as held values would be a small command step at every
@@ -462,10 +460,10 @@ pub fn simulate(
     out.insert("final_command_error".into(), json!(error));
     let flags = |v: &[bool]| -> Value {
         let m: Map<String, Value> = probe
-            .booleans
+            .boolean_names
             .iter()
             .zip(v)
-            .map(|((n, _), e)| (n.clone(), Value::Bool(*e)))
+            .map(|(n, e)| (n.clone(), Value::Bool(*e)))
             .collect();
         Value::Object(m)
     };
