@@ -308,8 +308,9 @@ fn tolerance_not_met(p: &Params, time: f64, step: f64, error: f64) -> StepError 
 
 /// [`fallback`], undone when a substep is unstable or the end non-finite: the fixed substeps
 /// cannot take a mode much stiffer than `1 / max_internal_step`, and there the
-/// error-controlled method, whose step size follows the stability limit, must go on instead. The peaks, the validity record and the counts are restored; `None`
-/// says the fallback was refused. (An observer of the step has seen the refused points.)
+/// error-controlled method, whose step size follows the stability limit, must go on instead.
+/// The peaks, the validity record and the counts are restored; `None` says the fallback was
+/// refused. (An observer of the step has seen the refused points.)
 #[allow(clippy::too_many_arguments)]
 fn guarded_fallback<O: Observer, const K: u8>(
     f: &StepRhs<'_, O, K>,

@@ -171,7 +171,7 @@ impl Model {
                     && same_inputs(&e.inputs, &self.inputs) =>
             {
                 let mut out = e.out;
-                out.validity = Limits::of(&self.params).check(&Sample::of(&out, self.inputs.vx));
+                crate::rhs::with_validity(&self.params, &self.inputs, &mut out);
                 out
             }
             _ => evaluate(&self.params, &self.inputs, &self.x).1,

@@ -49,8 +49,14 @@ pub fn evaluate(p: &Params, u: &Inputs, x: &State) -> (State, Outputs) {
         ActuatorKind::FlowLimited => evaluate_as::<FLOW_LIMITED>(p, u, x),
         ActuatorKind::Valve => evaluate_as::<VALVE>(p, u, x),
     };
-    out.validity = Limits::of(p).check(&Sample::of(&out, u.vx));
+    with_validity(p, u, &mut out);
     (dx, out)
+}
+
+/// Sets the validity conditions of `out`, outputs at inputs `u` ([`evaluate`] leaves them to
+/// this, and so does a step's reused end evaluation).
+pub(crate) fn with_validity(p: &Params, u: &Inputs, out: &mut Outputs) {
+    out.validity = Limits::of(p).check(&Sample::of(out, u.vx));
 }
 
 /// [`evaluate`] for the actuator kind `K`, without the validity conditions.
